@@ -1,0 +1,55 @@
+"""Compare the measured series of two result files, e.g. the same case on CPU and CUDA.
+
+    python -m benchmarks.compare_results cpu/result.h5 cuda/result.h5
+
+For each measured series this prints the largest difference over the run relative to the
+series' scale (its largest magnitude in the reference) and the relative difference of the
+final value. Series are compared at equal sample times; both runs must have written them at
+the same output times (same scenario and output interval), otherwise the comparison stops
+with a message. The time step is computed on the device from the state, so two devices may
+take slightly different steps: samples are matched by time, not by step index.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from warp_spray.io import read_result
+
+TIME_MATCH_NS = 1e-3  # output times are multiples of the interval; a mismatch above this is a different schedule
+
+
+def compare(ref_path: str, other_path: str) -> list[tuple[str, float, float]]:
+    """(name, max |diff| / max |ref|, |final diff| / max |ref|) for every common series."""
+    ref, oth = read_result(ref_path, load_fields=False), read_result(other_path, load_fields=False)
+    rows = []
+    for name in sorted(set(ref["series"]) & set(oth["series"])):
+        a, b = ref["series"][name], oth["series"][name]
+        n = min(len(a["time"]), len(b["time"]))
+        if n == 0:
+            continue
+        if np.abs(a["time"][:n] - b["time"][:n]).max() > TIME_MATCH_NS:
+            sys.exit(f"compare_results: series {name!r} was sampled at different times in the two files")
+        va, vb = a["value"][:n], b["value"][:n]
+        scale = float(np.abs(va).max()) or 1.0
+        rows.append((name, float(np.abs(va - vb).max()) / scale, float(abs(va[-1] - vb[-1])) / scale))
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("reference")
+    ap.add_argument("other")
+    args = ap.parse_args(argv)
+    rows = compare(args.reference, args.other)
+    print("| series | max diff / scale | final diff / scale |\n|---|---|---|")
+    for name, worst, final in rows:
+        print(f"| {name} | {worst:.2e} | {final:.2e} |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
