@@ -72,10 +72,13 @@ def test_quarter_3d_agrees_with_axisymmetric(tmp_path, cells):
     """Same impact, two formulations (issue 3): crater ratio and the peak of the mean
     interface temperature within 5 %, final kinetic energy within 5 % of the initial.
 
-    The peak of the *maximum* interface temperature is an extreme over 13x more points
-    in 3D (a Cartesian lattice samples the interface ring at every azimuth): it is 7.5 %
-    higher at 16 cells per diameter, 11 % at 10, so it converges but is not asserted at
-    this CPU-affordable resolution.
+    The peak of the *maximum* interface temperature is not asserted. It is an extreme
+    over about 17x more interface points in 3D, where each ring of the axisymmetric run
+    is sampled at every azimuth: 3D is 11 % higher at 10 cells per diameter, 7.5 % at 16
+    and 8.0 % at 24. The ring averages agree: at 24 cells and 20 ns the mean interface
+    temperature in 2 um radial bins differs by at most 3.7 % between the two, with no
+    trend between lattice axes and diagonals, while the scatter within a bin (std up to
+    110 K) gives the larger 3D sample the higher maximum.
     """
     kw = dict(r=40.0, h=30.0, cells=cells, end=20.0)
     a = _run(tmp_path, geometry="axisymmetric", **kw)
