@@ -7,15 +7,15 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT
 small="--set numerics.geometry=3d-quarter --set numerics.cells_per_diameter=8 --set target.radius_um=30
        --set target.height_um=24 --set numerics.end_time_ns=40 --set output.interval_ns=2 --set output.rrd=false"
 # 1. the small case of the CPU-vs-CUDA comparison (its CPU twin: the same command with --device cpu)
-timeout 80 python3 -m warp_spray.cli run scenarios/quick.toml --device cuda --out /tmp/small --quiet $small \
+timeout 120 python3 -m warp_spray.cli run scenarios/quick.toml --device cuda --out /tmp/small --quiet $small \
   > "$OUT/small_cuda.txt" 2>&1; cp /tmp/small/result.h5 "$OUT/small_cuda.h5"; tail -25 "$OUT/small_cuda.txt"
 # 2. cost growth with resolution, with the MLS-MPM yardstick
-timeout 70 python3 -m benchmarks.bench_3d --device cuda --cells 20 30 50 --steps 20 2>&1 | tee "$OUT/bench_3d.md"
+timeout 150 python3 -m benchmarks.bench_3d --device cuda --cells 20 30 50 --steps 50 2>&1 | tee "$OUT/bench_3d.md"
 # 3. the default Ti-6Al-4V impact in 3D quarter geometry at 50 cells per diameter, end to end
 # (progress every 10 % shows the rate; SIGINT at the limit suspends with a checkpoint)
-timeout -s INT 120 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda --out /tmp/ti64_3d \
+timeout -s INT 240 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda --out /tmp/ti64_3d \
   --set numerics.geometry=3d-quarter --set output.rrd=false --set output.interval_ns=10 \
   > "$OUT/ti64_3d_cuda.txt" 2>&1; tail -28 "$OUT/ti64_3d_cuda.txt"
 # 4. the axisymmetric default on the same card
-timeout 30 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda --out /tmp/axi --quiet \
+timeout 60 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda --out /tmp/axi --quiet \
   --set output.rrd=false > "$OUT/ti64_axi_cuda.txt" 2>&1; tail -4 "$OUT/ti64_axi_cuda.txt"
