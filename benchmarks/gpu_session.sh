@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The GPU runs recorded in BENCHMARKS.md, as run on the lent machine after
-# `source .gpu/b/setup.sh` (see ../shared/gpu/README.md). Writes logs to $OUT.
+# The GPU runs recorded in BENCHMARKS.md, on the lent machine. Writes logs to $OUT.
+# One call (Warp packed by `python benchmarks/pack_warp_one.py`, carry [".gpu/one"]):
+#   source benchmarks/gpu_setup_one.sh && bash benchmarks/gpu_session.sh
+# or the two-call way of ../shared/gpu/README.md, ending in `source .gpu/b/setup.sh && ...`.
 set -uo pipefail
 export PYTHONPATH=$PWD:${PYTHONPATH:-} PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
