@@ -29,6 +29,9 @@ def compare(ref_path: str, other_path: str) -> list[tuple[str, float, float]]:
     for name in sorted(set(ref["series"]) & set(oth["series"])):
         a, b = ref["series"][name], oth["series"][name]
         n = min(len(a["time"]), len(b["time"]))
+        if len(a["time"]) != len(b["time"]):
+            print(f"compare_results: {name!r} has {len(a['time'])} and {len(b['time'])} samples; "
+                  f"comparing the first {n}", file=sys.stderr)
         if n == 0:
             continue
         if np.abs(a["time"][:n] - b["time"][:n]).max() > TIME_MATCH_NS:
