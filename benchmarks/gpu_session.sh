@@ -3,21 +3,28 @@
 # One call (Warp packed by `python benchmarks/pack_warp_one.py`, carry [".gpu/one"]):
 #   source benchmarks/gpu_setup_one.sh && bash benchmarks/gpu_session.sh
 # or the two-call way of ../shared/gpu/README.md, ending in `source .gpu/b/setup.sh && ...`.
+# The runs go shortest first; the 3D default at 50 cells/d_p gets whatever is left of
+# BUDGET_S (default 570 s, inside the device's 600 s per call). If it does not finish, it
+# suspends with a checkpoint and `bash benchmarks/gpu_resume.sh` on the still-warm machine
+# continues it.
 set -uo pipefail
 export PYTHONPATH=$PWD:${PYTHONPATH:-} PYTHONUNBUFFERED=1
+budget_s=${BUDGET_S:-570}
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
 small="--set numerics.geometry=3d-quarter --set numerics.cells_per_diameter=8 --set target.radius_um=30
        --set target.height_um=24 --set numerics.end_time_ns=40 --set output.interval_ns=2 --set output.rrd=false"
 # 1. the small case of the CPU-vs-CUDA comparison (its CPU twin: the same command with --device cpu)
 timeout 120 python3 -m warp_spray.cli run scenarios/quick.toml --device cuda --out /tmp/small --quiet $small \
   > "$OUT/small_cuda.txt" 2>&1; cp /tmp/small/result.h5 "$OUT/small_cuda.h5"; tail -25 "$OUT/small_cuda.txt"
-# 2. cost growth with resolution, with the MLS-MPM yardstick
-timeout 150 python3 -m benchmarks.bench_3d --device cuda --cells 20 30 50 --steps 50 2>&1 | tee "$OUT/bench_3d.md"
-# 3. the default Ti-6Al-4V impact in 3D quarter geometry at 50 cells per diameter, end to end
-# (progress every 10 % shows the rate; SIGINT at the limit suspends with a checkpoint)
-timeout -s INT 240 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda --out /tmp/ti64_3d \
-  --set numerics.geometry=3d-quarter --set output.rrd=false --set output.interval_ns=10 \
-  > "$OUT/ti64_3d_cuda.txt" 2>&1; tail -28 "$OUT/ti64_3d_cuda.txt"
-# 4. the axisymmetric default on the same card
+# 2. the axisymmetric default on the same card
 timeout 60 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda --out /tmp/axi --quiet \
   --set output.rrd=false > "$OUT/ti64_axi_cuda.txt" 2>&1; tail -4 "$OUT/ti64_axi_cuda.txt"
+# 3. cost growth with resolution, with the MLS-MPM yardstick
+timeout 150 python3 -m benchmarks.bench_3d --device cuda --cells 20 30 50 --steps 50 2>&1 | tee "$OUT/bench_3d.md"
+# 4. the default Ti-6Al-4V impact in 3D quarter geometry at 50 cells per diameter, end to end
+# (progress every 10 % shows the rate; SIGINT at the limit suspends with a checkpoint)
+left_s=$(( budget_s - SECONDS ))
+echo "3D default: ${left_s} s left of ${budget_s} s"
+timeout -s INT -k 25 $(( left_s - 25 )) python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda \
+  --out /tmp/ti64_3d --set numerics.geometry=3d-quarter --set output.rrd=false --set output.interval_ns=10 \
+  > "$OUT/ti64_3d_cuda.txt" 2>&1; echo "3D default exit code $?"; tail -28 "$OUT/ti64_3d_cuda.txt"
