@@ -8,6 +8,12 @@ final value. Series are compared at equal sample times; both runs must have writ
 the same output times (same scenario and output interval), otherwise the comparison stops
 with a message. The time step is computed on the device from the state, so two devices may
 take slightly different steps: samples are matched by time, not by step index.
+
+What "equal within float32 tolerance" means for a whole plastic impact depends on how much
+the run amplifies round-off. `--baseline B.h5` adds that yardstick: B is the reference case
+rerun on the same device with the impact velocity changed in its last float32 digit
+(e.g. 900 -> 900.0001 m/s, 1.1e-7 relative), and its column shows the spread one ulp of
+input produces. A device difference well inside a small multiple of it is round-off.
 """
 
 from __future__ import annotations
@@ -46,11 +52,20 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("reference")
     ap.add_argument("other")
+    ap.add_argument("--baseline", metavar="B.h5",
+                    help="the reference rerun with a one-ulp input change, for the round-off spread")
     args = ap.parse_args(argv)
     rows = compare(args.reference, args.other)
-    print("| series | max diff / scale | final diff / scale |\n|---|---|---|")
+    if args.baseline is None:
+        print("| series | max diff / scale | final diff / scale |\n|---|---|---|")
+        for name, worst, final in rows:
+            print(f"| {name} | {worst:.2e} | {final:.2e} |")
+        return 0
+    spread = {name: worst for name, worst, _ in compare(args.reference, args.baseline)}
+    print("| series | max diff / scale | final diff / scale | one-ulp spread (max) |\n|---|---|---|---|")
     for name, worst, final in rows:
-        print(f"| {name} | {worst:.2e} | {final:.2e} |")
+        base = f"{spread[name]:.2e}" if name in spread else "-"
+        print(f"| {name} | {worst:.2e} | {final:.2e} | {base} |")
     return 0
 
 
