@@ -25,6 +25,7 @@ timeout 150 python3 -m benchmarks.bench_3d --device cuda --cells 20 30 50 --step
 # (progress every 10 % shows the rate; SIGINT at the limit suspends with a checkpoint)
 left_s=$(( budget_s - SECONDS ))
 echo "3D default: ${left_s} s left of ${budget_s} s"
+if [ "$left_s" -lt 90 ]; then echo "3D default: skipped, too little time left"; exit 0; fi
 timeout -s INT -k 25 $(( left_s - 25 )) python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda \
   --out /tmp/ti64_3d --set numerics.geometry=3d-quarter --set output.rrd=false --set output.interval_ns=10 \
   > "$OUT/ti64_3d_cuda.txt" 2>&1; echo "3D default exit code $?"; tail -28 "$OUT/ti64_3d_cuda.txt"
