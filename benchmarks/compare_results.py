@@ -56,11 +56,17 @@ def main(argv: list[str] | None = None) -> int:
                     help="the reference rerun with a one-ulp input change, for the round-off spread")
     args = ap.parse_args(argv)
     rows = compare(args.reference, args.other)
-    if args.baseline is None:
-        print("| series | max diff / scale | final diff / scale |\n|---|---|---|")
-        for name, worst, final in rows:
-            print(f"| {name} | {worst:.2e} | {final:.2e} |")
-        return 0
+    spread = None if args.baseline is None else {n: w for n, w, _ in compare(args.reference, args.baseline)}
+    head, rule = "| series | max diff / scale | final diff / scale |", "|---|---|---|"
+    if spread is not None:
+        head, rule = head + " one-ulp spread (max) |", rule + "---|"
+    print(head + "\n" + rule)
+    for name, worst, final in rows:
+        line = f"| {name} | {worst:.2e} | {final:.2e} |"
+        if spread is not None:
+            line += f" {spread[name]:.2e} |" if name in spread else " - |"
+        print(line)
+    return 0
     spread = {name: worst for name, worst, _ in compare(args.reference, args.baseline)}
     print("| series | max diff / scale | final diff / scale | one-ulp spread (max) |\n|---|---|---|---|")
     for name, worst, final in rows:

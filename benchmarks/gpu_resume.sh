@@ -4,7 +4,4 @@
 set -uo pipefail
 export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
 [ -f /tmp/ti64_3d/checkpoint.h5 ] || { echo "gpu_resume.sh: no /tmp/ti64_3d/checkpoint.h5 (fresh machine?)" >&2; exit 1; }
-timeout -s INT -k 25 $(( ${BUDGET_S:-570} - 25 )) python3 -m warp_spray.cli run scenarios/ti64-900.toml \
-  --device cuda --out /tmp/ti64_3d --resume --set numerics.geometry=3d-quarter --set output.rrd=false \
-  --set output.interval_ns=10 > "$OUT/ti64_3d_cuda_resumed.txt" 2>&1
-echo "3D default (resumed) exit code $?"; tail -28 "$OUT/ti64_3d_cuda_resumed.txt"
+bash benchmarks/gpu_3d_default.sh "${BUDGET_S:-570}" "$OUT/ti64_3d_cuda_resumed.txt" --resume

@@ -22,10 +22,4 @@ timeout 60 python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda -
 # 3. cost growth with resolution, with the MLS-MPM yardstick
 timeout 150 python3 -m benchmarks.bench_3d --device cuda --cells 20 30 50 --steps 50 2>&1 | tee "$OUT/bench_3d.md"
 # 4. the default Ti-6Al-4V impact in 3D quarter geometry at 50 cells per diameter, end to end
-# (progress every 10 % shows the rate; SIGINT at the limit suspends with a checkpoint)
-left_s=$(( budget_s - SECONDS ))
-echo "3D default: ${left_s} s left of ${budget_s} s"
-if [ "$left_s" -lt 90 ]; then echo "3D default: skipped, too little time left"; exit 0; fi
-timeout -s INT -k 25 $(( left_s - 25 )) python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda \
-  --out /tmp/ti64_3d --set numerics.geometry=3d-quarter --set output.rrd=false --set output.interval_ns=10 \
-  > "$OUT/ti64_3d_cuda.txt" 2>&1; echo "3D default exit code $?"; tail -28 "$OUT/ti64_3d_cuda.txt"
+bash benchmarks/gpu_3d_default.sh $(( budget_s - SECONDS )) "$OUT/ti64_3d_cuda.txt"
