@@ -8,6 +8,6 @@ limit_s=$1 log=$2; shift 2
 echo "3D default: ${limit_s} s available"
 if [ "$limit_s" -lt 90 ]; then echo "3D default: skipped, too little time left"; exit 0; fi
 timeout -s INT -k 25 $(( limit_s - 25 )) python3 -m warp_spray.cli run scenarios/ti64-900.toml --device cuda \
-  --out /tmp/ti64_3d --set numerics.geometry=3d-quarter --set output.rrd=false --set output.interval_ns=10 "$@" \
+  --out /tmp/ti64_3d --set numerics.geometry=3d-quarter --set output.rrd=false --set output.snapshot_every=10 "$@" \
   > "$log" 2>&1
 echo "3D default exit code $?"; tail -28 "$log"

@@ -61,6 +61,25 @@ def test_recording_reads_back(quick_run):
     assert any(p.startswith("/series/crater_ratio") for p in paths)
 
 
+def test_sparse_snapshots_keep_every_measurement(quick_run, tmp_path):
+    """output.snapshot_every = 4: fields at outputs 0, 4, 8, ... and at the end, the series at
+    every output. Writing fewer snapshots must not touch the solution: on the CPU (deterministic
+    kernels) series and the shared snapshots are bit-identical to the every-output run."""
+    _, dense_out = quick_run
+    out = tmp_path / "sparse"
+    assert main(["run", str(QUICK), "--device", "cpu", "--out", str(out), "--quiet",
+                 "--set", "output.snapshot_every=4", "--set", "output.rrd=false"]) == 0
+    dense, sparse = read_result(dense_out / "result.h5"), read_result(out / "result.h5")
+    n_out = len(dense["series"]["crater_ratio"]["value"])
+    expected = sorted({*range(0, n_out, 4), n_out - 1})
+    assert [s["step"] for s in sparse["snapshots"]] == [dense["snapshots"][i]["step"] for i in expected]
+    for name in REQUIRED_SERIES:
+        np.testing.assert_array_equal(sparse["series"][name]["value"], dense["series"][name]["value"])
+    for snap, i in zip(sparse["snapshots"], expected):
+        for f in SNAPSHOT_FIELDS:
+            np.testing.assert_array_equal(snap["fields"][f], dense["snapshots"][i]["fields"][f])
+
+
 @pytest.mark.parametrize("args, key", [
     (["--set", "projectile.velocity_m_s=-5"], "projectile.velocity_m_s"),
     (["--set", "numerics.cells_per_diameter=2"], "numerics.cells_per_diameter"),

@@ -210,6 +210,8 @@ def run_scenario(scn, opts: RunOptions) -> RunResult:
     nm = scn.numerics
     interval = scn.output.interval_ns
     end = nm.end_time_ns
+    t_stop = end - 1e-9 * interval   # the run ends at the first output at or after this
+    snapshot_every = scn.output.snapshot_every
     limit = RUNAWAY_SPEED_FACTOR * (sim.model.wave_speed + sim.model.host["v0"])
     cfl_h = sim.model.cfl * sim.model.grid.h
     t, step, dt, health = sim.clock_values()
@@ -229,7 +231,7 @@ def run_scenario(scn, opts: RunOptions) -> RunResult:
                           "code_version": warp_spray.__version__})
 
     try:
-        while t < end - 1e-9 * interval:
+        while t < t_stop:
             t_next = min(next_out_index * interval, end)
             n = max(1, min(nm.health_check_interval_steps, math.ceil((t_next - t) / dt - 1e-6)))
             sim.advance(n)
@@ -241,7 +243,7 @@ def run_scenario(scn, opts: RunOptions) -> RunResult:
                     f"last good state kept at step {int(sim.last_good[1].step.numpy()[0])}")
             sim.remember_good()
             if t >= t_next - 1e-6 * dt:
-                outputs.record(step, t)
+                outputs.record(step, t, with_snapshot=t >= t_stop or next_out_index % snapshot_every == 0)
                 next_out_index = int(math.floor(t / interval + 1e-6)) + 1
             if next_ckpt is not None and step >= next_ckpt:
                 write_ckpt(step, t)

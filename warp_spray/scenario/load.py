@@ -86,6 +86,7 @@ class NumericsSpec:
 @dataclass(frozen=True)
 class OutputSpec:
     interval_ns: float  # [ns]
+    snapshot_every: int  # particle fields at every N-th output time, and at the last
     rrd: bool
     color_by: str  # "temperature" | "eps_p" | "von_mises" | "body"
     revolve: bool

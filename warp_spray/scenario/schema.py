@@ -350,8 +350,13 @@ SCENARIO_FIELDS: tuple[Field, ...] = (
           pattern_doc='one of "auto", "cpu", "cuda" or "cuda:N"'),
     # output
     Field("output.interval_ns", "float",
-          "time between particle snapshots and rerun frames (<= numerics.end_time_ns)",
+          "time between measurements (the series) and, unless snapshot_every > 1, between "
+          "snapshots (<= numerics.end_time_ns)",
           unit="ns", gt=0, le=1e5),
+    Field("output.snapshot_every", "int",
+          "write the particle fields (HDF5 snapshot, rerun frame) at every N-th output time and "
+          "at the last; the measurements are taken at every output time",
+          default=1, ge=1, le=1_000_000),
     Field("output.rrd", "bool", "save a rerun recording (.rrd)", default=True),
     Field("output.color_by", "str", "field that colors the rerun points",
           default="temperature", choices=("temperature", "eps_p", "von_mises", "body")),
