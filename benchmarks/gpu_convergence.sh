@@ -5,8 +5,8 @@
 # One call, after Warp is there:
 #   source benchmarks/gpu_setup_one.sh && bash benchmarks/gpu_convergence.sh
 # Runs in order of value and skips what no longer fits BUDGET_S (default 570 s): the 3D
-# default (Ti-6Al-4V, 50 cells/d_p), then axisymmetric 20-200 cells/d_p, 3D 20 and 30,
-# the CP-Ti 3D default, 3D 70. Logs: $OUT/conv_<geometry>_<material>_<cells>.txt.
+# default (Ti-6Al-4V, 50 cells/d_p), 3D 20 and 30, axisymmetric at AXI_CELLS (default
+# 20-200 cells/d_p), 3D 70, the CP-Ti 3D default. Logs: $OUT/conv_<geometry>_<material>_<cells>.txt.
 set -uo pipefail
 export PYTHONPATH=$PWD:${PYTHONPATH:-} PYTHONUNBUFFERED=1
 budget_s=${BUDGET_S:-570}
@@ -26,8 +26,8 @@ run() {
 
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
 run scenarios/ti64-900.toml 3d-quarter 50 180   # first: includes compiling the kernels
-for c in 20 30 50 70 100 140 200; do run scenarios/ti64-900.toml axisymmetric "$c" 60; done
 run scenarios/ti64-900.toml 3d-quarter 20 30
 run scenarios/ti64-900.toml 3d-quarter 30 40
-run scenarios/cp-ti-900.toml 3d-quarter 50 120
+for c in ${AXI_CELLS:-20 30 50 70 100 140 200}; do run scenarios/ti64-900.toml axisymmetric "$c" 60; done
 run scenarios/ti64-900.toml 3d-quarter 70 240
+run scenarios/cp-ti-900.toml 3d-quarter 50 120
