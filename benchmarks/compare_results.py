@@ -67,12 +67,6 @@ def main(argv: list[str] | None = None) -> int:
             line += f" {spread[name]:.2e} |" if name in spread else " - |"
         print(line)
     return 0
-    spread = {name: worst for name, worst, _ in compare(args.reference, args.baseline)}
-    print("| series | max diff / scale | final diff / scale | one-ulp spread (max) |\n|---|---|---|---|")
-    for name, worst, final in rows:
-        base = f"{spread[name]:.2e}" if name in spread else "-"
-        print(f"| {name} | {worst:.2e} | {final:.2e} | {base} |")
-    return 0
 
 
 if __name__ == "__main__":
