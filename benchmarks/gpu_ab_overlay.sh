@@ -6,7 +6,9 @@
 # (each file goes to the path of the same name in the tree; a name found twice is an error),
 # then one call with carry [".gpu/one", ".gpu/ab"] and the command
 #   source benchmarks/gpu_setup_one.sh && bash benchmarks/gpu_ab_overlay.sh
-# Env: DEVICE (cuda; cpu for a dry run here), OVERLAY (default .gpu/ab), SCENARIO (scenarios/ti64-900.toml), STEPS (2000), REPS (2,
+# Or B is a committed patch against this tree (survives a fresh checkout; no carry needed):
+#   PATCH=benchmarks/ab/tiled-clock.patch bash benchmarks/gpu_ab_overlay.sh
+# Env: PATCH (a patch file for B instead of OVERLAY), DEVICE (cuda; cpu for a dry run here), OVERLAY (default .gpu/ab), SCENARIO (scenarios/ti64-900.toml), STEPS (2000), REPS (2,
 # A and B alternating), EXTRA (more bench_impact arguments, e.g. "--set numerics.geometry=3d-quarter").
 # Prints each bench_impact line with its tree; B's output also lands in $OUT/ab.txt.
 set -uo pipefail
@@ -16,12 +18,14 @@ steps=${STEPS:-2000}
 reps=${REPS:-2}
 b=/tmp/ab-tree
 rm -rf "$b" && mkdir -p "$b" && cp -r kernels warp_spray benchmarks scenarios pyproject.toml "$b"/ || exit 1
-for f in "$overlay"/*; do
+if [ -n "${PATCH:-}" ]; then
+  (cd "$b" && git apply "$OLDPWD/$PATCH") && echo "B: $PATCH applied" || { echo "gpu_ab_overlay.sh: $PATCH does not apply" >&2; exit 2; }
+else for f in "$overlay"/*; do
   name=$(basename "$f")
   mapfile -t hits < <(cd "$b" && find kernels warp_spray benchmarks -name "$name" -type f)
   [ "${#hits[@]}" -eq 1 ] || { echo "gpu_ab_overlay.sh: $name matches ${#hits[@]} files in the tree" >&2; exit 2; }
   cp "$f" "$b/${hits[0]}" && echo "B: ${hits[0]} from $f"
-done
+done; fi
 for r in $(seq "$reps"); do
   for tree in "$PWD" "$b"; do
     tag=A; [ "$tree" = "$b" ] && tag=B
