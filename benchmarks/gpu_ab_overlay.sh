@@ -8,7 +8,8 @@
 #   source benchmarks/gpu_setup_one.sh && bash benchmarks/gpu_ab_overlay.sh
 # Or B is a committed patch against this tree (survives a fresh checkout; no carry needed):
 #   PATCH=benchmarks/ab/tiled-clock.patch bash benchmarks/gpu_ab_overlay.sh
-# Env: PATCH (a patch file for B instead of OVERLAY), DEVICE (cuda; cpu for a dry run here), OVERLAY (default .gpu/ab), SCENARIO (scenarios/ti64-900.toml), STEPS (2000), REPS (2,
+# Env: PATCH (a patch file for B instead of OVERLAY), COMPARE (set: also the quick case in A and B,
+# compared within the one-ulp spread), DEVICE (cuda; cpu for a dry run here), OVERLAY (default .gpu/ab), SCENARIO (scenarios/ti64-900.toml), STEPS (2000), REPS (2,
 # A and B alternating), EXTRA (more bench_impact arguments, e.g. "--set numerics.geometry=3d-quarter").
 # Prints each bench_impact line with its tree; B's output also lands in $OUT/ab.txt.
 set -uo pipefail
@@ -34,3 +35,13 @@ for r in $(seq "$reps"); do
       --steps "$steps" ${EXTRA:-} 2>&1 | tail -n 4) | tee -a "${OUT:-/tmp}/ab.txt"
   done
 done
+if [ -n "${COMPARE:-}" ]; then   # the quick case on this device in A and B: do the results agree to round-off?
+  for tree in "$PWD" "$b"; do
+    (cd "$tree" && PYTHONPATH=/tmp/site:$tree python3 -m warp_spray.cli run scenarios/quick.toml --device "${DEVICE:-cuda}" \
+      --set output.rrd=false --out "/tmp/ab-quick/$(basename "$tree")" --force --quiet > /dev/null 2>&1) || echo "quick case failed in $tree"
+  done
+  (cd "$PWD" && PYTHONPATH=/tmp/site:$PWD python3 -m warp_spray.cli run scenarios/quick.toml --device "${DEVICE:-cuda}" \
+    --set output.rrd=false --set projectile.velocity_m_s=900.0001 --out /tmp/ab-quick/ulp --force --quiet > /dev/null 2>&1)
+  PYTHONPATH=/tmp/site:$PWD python3 -m warp_spray.cli compare "/tmp/ab-quick/$(basename "$PWD")/result.h5" \
+    "/tmp/ab-quick/$(basename "$b")/result.h5" --baseline /tmp/ab-quick/ulp/result.h5 2>&1 | tee -a "${OUT:-/tmp}/ab.txt"
+fi

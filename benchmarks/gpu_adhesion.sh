@@ -98,6 +98,12 @@ elif [ "$plan" = bound ]; then
   search ti64-film-100 $BF 500 1000 20 "${U[@]}" "${c100[@]}"
   search cpti-100 $C 600 1200 25 "${U[@]}" "${c100[@]}"
   search ti64-50 $B 500 900 10 "${U[@]}" "${c50[@]}"
+elif [ "$plan" = bound200 ]; then   # after PLAN=bound (2026-12-21): 200 cells/d_p held Ti-6Al-4V at 640-730 m/s
+  U=(--set adhesion.separation_law=unbreakable)
+  for v in 500 560 600 625; do probe ti64-200-scan2/v-$v $B $v "${U[@]}" --set numerics.cells_per_diameter=200; done
+  for v in 620 670 710 740; do probe cpti-200-scan/v-$v $C $v "${U[@]}" --set numerics.cells_per_diameter=200; done
+  # the outcome near the 50 cells/d_p bound is not monotone in v (700 adhered, 718.75 undecided, 734.38 adhered)
+  for v in 705 712.5 725 729; do probe ti64-50-band/v-$v $B $v "${U[@]}" "${c50[@]}"; done
 fi
 wait
 python3 -m benchmarks.adhesion_table "$OUT/searches" > "$OUT/summary.md" 2>> "$log"
