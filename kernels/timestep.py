@@ -28,20 +28,25 @@ def advance_clock(
     stripes: wp.array2d(dtype=float),   # partial energy sums of the step; folded into diag, reset
     diag: wp.array(dtype=float),
 ):
-    time[0] = time[0] + wp.float64(dt[0])
-    step[0] = step[0] + wp.int64(1)
-    v2 = float(0.0)
-    for s in range(N_STRIPES):
-        v2 = wp.max(v2, vmax2[s])
-        vmax2[s] = 0.0
+    """One block folds the N_STRIPES partial sums with tile reductions (launch_tiled, dim=[1],
+    block_dim=N_STRIPES); lane 0 then writes the clock. On the CPU the block is one thread and
+    the reductions run in stripe order, as the serial loop did."""
+    _blk, lane = wp.tid()
+    v2 = wp.tile_max(wp.tile_load(vmax2, shape=N_STRIPES))[0]
+    acc = wp.vector(dtype=float, length=N_STRIPED)
     for slot in range(N_STRIPED):
-        acc = float(0.0)
-        for s in range(N_STRIPES):
-            acc += stripes[slot, s]
-            stripes[slot, s] = 0.0
-        diag[STRIPED[slot]] = diag[STRIPED[slot]] + acc
-    dt[0] = wp.min(cfl * h / (wave_speed + wp.sqrt(v2)), dt_max)
-    diag[DIAG_FORCE] = diag[DIAG_FORCE_STEP]
-    diag[DIAG_RADIUS] = diag[DIAG_RADIUS_STEP]
-    diag[DIAG_FORCE_STEP] = 0.0
-    diag[DIAG_RADIUS_STEP] = 0.0
+        acc[slot] = wp.tile_sum(wp.tile_load(stripes, shape=(1, N_STRIPES), offset=(slot, 0)))[0]
+    # every lane has read its stripes (the reductions synchronise the block) before any is reset
+    wp.tile_store(vmax2, wp.tile_zeros(shape=N_STRIPES, dtype=float))
+    for slot in range(N_STRIPED):
+        wp.tile_store(stripes, wp.tile_zeros(shape=(1, N_STRIPES), dtype=float), offset=(slot, 0))
+    if lane == 0:
+        time[0] = time[0] + wp.float64(dt[0])
+        step[0] = step[0] + wp.int64(1)
+        for slot in range(N_STRIPED):
+            diag[STRIPED[slot]] = diag[STRIPED[slot]] + acc[slot]
+        dt[0] = wp.min(cfl * h / (wave_speed + wp.sqrt(v2)), dt_max)
+        diag[DIAG_FORCE] = diag[DIAG_FORCE_STEP]
+        diag[DIAG_RADIUS] = diag[DIAG_RADIUS_STEP]
+        diag[DIAG_FORCE_STEP] = 0.0
+        diag[DIAG_RADIUS_STEP] = 0.0

@@ -151,7 +151,7 @@ class Solver:
             ])
         if self.adhesion is not None:
             self._bond_update(state_in, state_out, clock)
-        wp.launch(timestep.advance_clock, dim=1, device=dev, inputs=[
+        wp.launch_tiled(timestep.advance_clock, dim=[1], block_dim=N_STRIPES, device=dev, inputs=[
             m.cfl, m.grid.h, m.wave_speed, m.dt_max,
         ], outputs=[clock.time, clock.step, clock.dt, clock.vmax2, clock.stripes, clock.diag])
 
