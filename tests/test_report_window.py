@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from warp_spray.report.load import Result, Sweep
-from warp_spray.report.window import window_figure
+from warp_spray.report.window import panel_title, window_figure
 
 
 def _case(v: float, d: float, outcome: str | None, balance: float = 1.0) -> Result:
@@ -27,3 +27,12 @@ def test_window_draws_each_outcome_and_skips_sweeps_without_one(tmp_path):
     notes = []
     assert window_figure([Sweep("bare", tmp_path, {}, {"a": _case(600, 30, None)})], tmp_path, notes) is None
     assert any("no adhesion outcome" in n for n in notes)
+
+
+def test_panel_title_names_the_bond_law_and_resolution(tmp_path):
+    """A window of unbreakable bonds is titled as the formation bound; the default law as bilinear."""
+    case = _case(800, 30, "adhered")
+    case.params.update({"adhesion": {"separation_law": "unbreakable"}, "numerics": {"cells_per_diameter": 25}})
+    title = panel_title(Sweep("w", tmp_path, {}, {"a": case}))
+    assert title.splitlines() == ["Ti-6Al-4V, no film", "unbreakable bonds: the formation bound, 25 cells/d_p"]
+    assert panel_title(Sweep("w", tmp_path, {}, {"a": _case(800, 30, "adhered")})).splitlines()[1] == "bilinear bonds"

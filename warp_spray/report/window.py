@@ -4,8 +4,9 @@ Drawn from every sweep whose cases carry the adhesion outcome (warp_spray.measur
 adhered as filled circles, rebounded as crosses, undecided as open squares; an impact that
 erodes the target (warp_spray.vcrit.criteria.erosion: deposit balance <= 0) is ringed by a
 triangle, so the window runs from the first adhered velocity to the first eroding one. The
-label beside a point is its bonded fraction of the largest contact area. matplotlib,
-imported lazily."""
+label beside a point is its bonded fraction of the largest contact area; each panel's title
+names the bonds' separation law and the resolution, so a formation bound (unbreakable bonds,
+docs/bonding.md) is not read as a prediction. matplotlib, imported lazily."""
 
 from __future__ import annotations
 
@@ -19,6 +20,17 @@ VELOCITY, DIAMETER = "projectile.velocity_m_s", "projectile.diameter_um"
 STYLE = {"adhered": dict(marker="o", color="C2"), "rebounded": dict(marker="x", color="C3"),
          "undecided": dict(marker="s", color="0.5", facecolors="none")}
 ERODING = dict(marker="^", s=160, facecolors="none", edgecolors="C1", linewidths=1.5)
+
+
+LAW_TITLES = {"bilinear": "bilinear bonds", "unbreakable": "unbreakable bonds: the formation bound"}
+
+
+def panel_title(sw: Sweep) -> str:
+    """The sweep's label, then its bonds' separation law and cells/d_p (from its first case)."""
+    r = next(iter(sw.cases.values()))
+    law = r.value("adhesion.separation_law") or "bilinear"
+    cells = r.value("numerics.cells_per_diameter")
+    return f"{sw.label}\n{LAW_TITLES.get(law, law)}" + (f", {cells:g} cells/d_p" if isinstance(cells, (int, float)) else "")
 
 
 def window_figure(sweeps: list[Sweep], out: Path, notes: list[str]) -> Path | None:
@@ -48,7 +60,7 @@ def window_figure(sweeps: list[Sweep], out: Path, notes: list[str]) -> Path | No
             frac = r.summary.get("bonded_fraction_of_contact")
             if frac is not None:
                 ax.annotate(f"{frac:.2f}", (v, d), textcoords="offset points", xytext=(5, 5), fontsize=7)
-        ax.set(xlabel="impact velocity [m/s]", ylabel="particle diameter [um]", title=sw.label)
+        ax.set(xlabel="impact velocity [m/s]", ylabel="particle diameter [um]", title=panel_title(sw))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("deposition window: outcome of each impact (label: bonded fraction of the contact)")
