@@ -172,10 +172,22 @@ def node_positions(grid: Grid) -> np.ndarray:
     return o + grid.h * np.stack([i.ravel(), j.ravel(), l.ravel()], axis=1)
 
 
+def node_lattice_positions(grid: Grid) -> np.ndarray:
+    """node_positions with the origin put back on its lattice (a whole number of cells from
+    0 along each axis, make_grid) in float64, where grid.origin holds it rounded to float32:
+    for selecting node planes by position. The float32 origin can be off by more than any
+    tolerance small against h (a millionth of a cell is 3e-7 um at 100 cells/d_p and 30 um, the
+    float32 error of a 45 um origin 2e-6 um), which put the fixed bottom one node plane below
+    the substrate at some diameters and resolutions (e.g. 20 um at 25 cells/d_p)."""
+    i, j, l = np.meshgrid(np.arange(grid.nx), np.arange(grid.ny), np.arange(grid.nz), indexing="ij")
+    o = np.round(np.array(grid.origin, dtype=np.float64) / grid.h) * grid.h
+    return o + grid.h * np.stack([i.ravel(), j.ravel(), l.ravel()], axis=1)
+
+
 def boundary_masks(grid: Grid, geo: Geometry, n_bodies: int, planar: bool, has_wall: bool):
     """(FIX_* bits per body and node, node share, node distance from the axis)."""
-    nodes = node_positions(grid)
-    node_r = np.hypot(nodes[:, 0], nodes[:, 1])
+    node_r = np.hypot(*node_positions(grid)[:, :2].T)   # as the kernels place the nodes (float32 origin)
+    nodes = node_lattice_positions(grid)                  # for the planes: exact multiples of h
     eps = 1e-6 * geo.h
     share = np.ones(grid.n_nodes)
     bc = np.zeros((n_bodies, grid.n_nodes), dtype=np.int32)
@@ -192,7 +204,7 @@ def boundary_masks(grid: Grid, geo: Geometry, n_bodies: int, planar: bool, has_w
     if not has_wall:
         bottom = nodes[:, 2] <= -geo.substrate_height + eps
         bc[BODY_TARGET, bottom] |= int(FIX_X) | int(FIX_Y) | int(FIX_Z)  # fixed bottom
-        rollers = node_r >= geo.substrate_radius - eps
+        rollers = np.hypot(nodes[:, 0], nodes[:, 1]) >= geo.substrate_radius - eps
         bc[BODY_TARGET, rollers] |= int(FIX_R)  # cylindrical side on rollers
     return bc, share, node_r
 
