@@ -165,29 +165,25 @@ def make_grid(geo: Geometry, r_extent: float, z_low: float, z_high: float, mirro
     return grid
 
 
-def node_positions(grid: Grid) -> np.ndarray:
-    """(n_nodes, 3) node positions in flat order k = (i * ny + j) * nz + l."""
+def node_positions(grid: Grid, on_lattice: bool = False) -> np.ndarray:
+    """(n_nodes, 3) node positions in flat order k = (i * ny + j) * nz + l. With on_lattice, the
+    origin is put back on its lattice in float64 (a whole number of cells from 0 along each axis,
+    make_grid), where grid.origin holds it rounded to float32: for selecting node planes by
+    position. The float32 origin can be off by more than any tolerance small against h (a
+    millionth of a cell is 3e-7 um at 100 cells/d_p and 30 um, the float32 rounding of a 45 um
+    origin up to 3e-6 um), which put the fixed bottom one node plane below the substrate at some
+    diameters and resolutions (e.g. 20 um at 25 cells/d_p) until 2026-12-21."""
     i, j, l = np.meshgrid(np.arange(grid.nx), np.arange(grid.ny), np.arange(grid.nz), indexing="ij")
     o = np.array(grid.origin, dtype=np.float64)
-    return o + grid.h * np.stack([i.ravel(), j.ravel(), l.ravel()], axis=1)
-
-
-def node_lattice_positions(grid: Grid) -> np.ndarray:
-    """node_positions with the origin put back on its lattice (a whole number of cells from
-    0 along each axis, make_grid) in float64, where grid.origin holds it rounded to float32:
-    for selecting node planes by position. The float32 origin can be off by more than any
-    tolerance small against h (a millionth of a cell is 3e-7 um at 100 cells/d_p and 30 um, the
-    float32 error of a 45 um origin 2e-6 um), which put the fixed bottom one node plane below
-    the substrate at some diameters and resolutions (e.g. 20 um at 25 cells/d_p)."""
-    i, j, l = np.meshgrid(np.arange(grid.nx), np.arange(grid.ny), np.arange(grid.nz), indexing="ij")
-    o = np.round(np.array(grid.origin, dtype=np.float64) / grid.h) * grid.h
+    if on_lattice:
+        o = np.round(o / grid.h) * grid.h
     return o + grid.h * np.stack([i.ravel(), j.ravel(), l.ravel()], axis=1)
 
 
 def boundary_masks(grid: Grid, geo: Geometry, n_bodies: int, planar: bool, has_wall: bool):
     """(FIX_* bits per body and node, node share, node distance from the axis)."""
     node_r = np.hypot(*node_positions(grid)[:, :2].T)   # as the kernels place the nodes (float32 origin)
-    nodes = node_lattice_positions(grid)                  # for the planes: exact multiples of h
+    nodes = node_positions(grid, on_lattice=True)         # for the planes: exact multiples of h
     eps = 1e-6 * geo.h
     share = np.ones(grid.n_nodes)
     bc = np.zeros((n_bodies, grid.n_nodes), dtype=np.int32)
