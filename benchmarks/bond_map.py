@@ -33,9 +33,9 @@ def ring_areas(x: np.ndarray) -> np.ndarray:
     return x[:, 0] * 0.5 * np.linalg.norm(after - before, axis=1)
 
 
-def bond_map(path: str, bins: int) -> tuple[str, np.ndarray, np.ndarray, float, float]:
+def bond_map(path: str, bins: int, exposure: float | None) -> tuple[str, np.ndarray, np.ndarray, float, float]:
     """(label, share ever bonded per bin, share bonded at the peak per bin, particle radius,
-    the hemisphere's area share whose exposure ever passed EXPOSURE, or nan)."""
+    the hemisphere's area share whose exposure ever passed `exposure`, or nan without one)."""
     with h5py.File(path, "r", locking=False) as f:
         snaps = f["snapshots"]
         keys = sorted(snaps.keys())
@@ -44,12 +44,11 @@ def bond_map(path: str, bins: int) -> tuple[str, np.ndarray, np.ndarray, float, 
             raise SystemExit(f"{path}: no adhesion points (adhesion off)")
         material = first["material"][:]
         bond_material = int(material.max()) - 1   # bond points, then anchors (warp_spray.parts.bond_parts)
-        bonds = np.nonzero(material == bond_material)[0]
-        x0 = first["position"][:][bonds].astype(np.float64)
-        lower = x0[:, 2] < 0.5 * (x0[:, 2].min() + x0[:, 2].max())   # the hemisphere facing the substrate
-        bonds, r0 = bonds[lower], x0[lower, 0]
-        held = np.array([snaps[k]["bonded"][:][bonds] > 0 for k in keys])
         meridian = np.nonzero(material == bond_material)[0]   # all bond points, pole to pole
+        x0 = first["position"][:][meridian].astype(np.float64)
+        lower = x0[:, 2] < 0.5 * (x0[:, 2].min() + x0[:, 2].max())   # the hemisphere facing the substrate
+        bonds, r0 = meridian[lower], x0[lower, 0]
+        held = np.array([snaps[k]["bonded"][:][bonds] > 0 for k in keys])
         a0 = ring_areas(x0)
         y_max = np.zeros(len(meridian))
         for k in keys:
@@ -68,11 +67,8 @@ def bond_map(path: str, bins: int) -> tuple[str, np.ndarray, np.ndarray, float, 
     share_ever = np.bincount(which, ring * ever, bins) / np.where(total > 0, total, 1.0)
     share_peak = np.bincount(which, ring * held[peak], bins) / np.where(total > 0, total, 1.0)
     label = f"{path} ({len(bonds)} bond points below the equator, cell {h:.3g} um)"
-    exposed = float((ring * (y_max > EXPOSURE[0])).sum() / ring.sum()) if EXPOSURE else float("nan")
+    exposed = float((ring * (y_max > exposure)).sum() / ring.sum()) if exposure is not None else float("nan")
     return label, share_ever, share_peak, radius, exposed
-
-
-EXPOSURE: list[float] = []   # set from --exposure
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -81,9 +77,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--bins", type=int, default=10, help="bins of r0 from the axis to the particle's radius (default 10)")
     p.add_argument("--exposure", type=float, default=None, help="Bay's threshold exposure Y' for the exposed share")
     args = p.parse_args(argv)
-    if args.exposure is not None:
-        EXPOSURE[:] = [args.exposure]
-    maps = [bond_map(path, args.bins) for path in args.results]
+    maps = [bond_map(path, args.bins, args.exposure) for path in args.results]
     for i, (label, *_rest) in enumerate(maps):
         extra = f"; share whose exposure passed {args.exposure:g}: {maps[i][4]:.3f}" if args.exposure is not None else ""
         print(f"[{i}] {label}{extra}")
