@@ -18,6 +18,8 @@
 #                fixed velocities around the 100 cells/d_p bracket (640-700 m/s on the CPU after
 #                the bond points' fix of 2026-12-18); and the bilinear base cases (900 m/s, bare
 #                and with the film) at 200 cells/d_p, for the bonded area's convergence
+#   fixed200:    every 200 cells/d_p probe of bound and bound200 again after the supports' fix of
+#                ef5e3d6 (the fixed bottom one node plane low at 30 um, 200 cells/d_p)
 # Back in $OUT: gpu.txt, adhesion.log, one folder per search with its vcrit.json (probes'
 # result.h5 files stay on the machine), summary.md (python -m benchmarks.adhesion_table), and
 # probes.md: every search's and scan's probes with their bonded area, adhesion work per bonded
@@ -104,6 +106,13 @@ elif [ "$plan" = bound200 ]; then   # after PLAN=bound (2026-12-21): 200 cells/d
   for v in 620 670 710 740; do probe cpti-200-scan/v-$v $C $v "${U[@]}" --set numerics.cells_per_diameter=200; done
   # the outcome near the 50 cells/d_p bound is not monotone in v (700 adhered, 718.75 undecided, 734.38 adhered)
   for v in 705 712.5 725 729; do probe ti64-50-band/v-$v $B $v "${U[@]}" "${c50[@]}"; done
+elif [ "$plan" = fixed200 ]; then   # every 200 cells/d_p probe again after the supports' fix (ef5e3d6):
+  U=(--set adhesion.separation_law=unbreakable)   # at 30 um and 200 cells/d_p the bottom sat one plane low
+  c200=(--set numerics.cells_per_diameter=200)
+  for v in 450 500 530 560 600 625 670 730; do probe ti64-200-fixed/v-$v $B $v "${U[@]}" "${c200[@]}"; done
+  for v in 500 550 590 620 670 740; do probe cpti-200-fixed/v-$v $C $v "${U[@]}" "${c200[@]}"; done
+  probe ti64-bilinear-200-fixed/v-900 $B 900 "${c200[@]}"
+  probe ti64-film-bilinear-200-fixed/v-900 $BF 900 "${c200[@]}"
 fi
 wait
 python3 -m benchmarks.adhesion_table "$OUT/searches" > "$OUT/summary.md" 2>> "$log"
