@@ -132,6 +132,32 @@ def test_a_source_without_smtbq_is_refused_and_nothing_is_left(tmp_path):
     assert not prefix.exists() and not (tmp_path / "b.partial").exists()
 
 
+def test_what_pack_source_keeps_passes_the_source_check(tmp_path):
+    """A full tree (the required files plus folders a build does not need) packed as
+    --pack-source packs it is still a buildable source: the bundled {fmt} headers included
+    (on 2026-12-21 a pack without src/fmt failed to compile on a machine whose system fmt is
+    newer)."""
+    import shutil
+    full, packed = tmp_path / "full", tmp_path / "packed"
+    for rel in (*lb.REQUIRED_SOURCE, "src/fmt/core.h", "src/KOKKOS/kokkos.cpp", "doc/Manual.txt",
+                "potentials/unused.eam"):
+        (full / rel).parent.mkdir(parents=True, exist_ok=True)
+        (full / rel).write_text('#define LAMMPS_VERSION "29 Sep 2021"\n')
+    for m in lb.pack_members(full):
+        dst = packed / m.relative_to(full)
+        if m.is_dir():
+            shutil.copytree(m, dst)
+        elif m.exists():
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(m, dst)
+    assert lb.check_source(packed) == "29 Sep 2021"
+    assert (packed / "src" / "fmt" / "core.h").is_file()
+    assert not (packed / "src" / "KOKKOS").exists() and not (packed / "doc").exists()
+    shutil.rmtree(packed / "src" / "fmt")
+    with pytest.raises(UserInputError, match=r"missing src/fmt/format.h"):
+        lb.check_source(packed)
+
+
 def test_smtbq_needs_oxygen_as_type_1():
     """pair_smtbq takes parameters by position in pair_coeff and treats set 0 as O."""
     smtbq = Potential("smtbq", 0.0, 0.0, "/p", "/p/ffield.smtbq.TiO2")

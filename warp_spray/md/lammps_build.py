@@ -53,7 +53,9 @@ LAMMPS_PACKAGES = ("KSPACE", "MANYBODY", "QEQ", "SMTBQ")
 POTENTIAL_FILES = ("ffield.smtbq.TiO2", "ffield.comb3")
 SMTBQ_FILE = "ffield.smtbq.TiO2"
 # what a source tree must hold to be built here (relative paths)
-REQUIRED_SOURCE = ("cmake/CMakeLists.txt", "src/version.h", "src/SMTBQ/pair_smtbq.cpp",
+# (src/fmt: the {fmt} headers LAMMPS bundles; without them the compiler takes whatever fmt the
+# system has, and a newer one fails: `make_args_checked` is not a member of `fmt`)
+REQUIRED_SOURCE = ("cmake/CMakeLists.txt", "src/version.h", "src/fmt/format.h", "src/SMTBQ/pair_smtbq.cpp",
                    "python/lammps/core.py", f"potentials/{SMTBQ_FILE}")
 
 
@@ -328,9 +330,16 @@ def _build_in(prefix: Path, stage: Path, work: Path, jobs: int, source: Path | N
     return LammpsBuild(prefix, info)
 
 
-# what --pack-source keeps: the top of src/, the packages built here, MPI stubs, the cmake
-# build, the Python module, the potential files, the licence
-PACK_DIRS = ("cmake", "python", *(f"src/{p}" for p in ("STUBS", *LAMMPS_PACKAGES)))
+# what --pack-source keeps: the top of src/, the bundled {fmt} headers, the packages built here,
+# MPI stubs, the cmake build, the Python module, the potential files, the licence
+PACK_DIRS = ("cmake", "python", *(f"src/{p}" for p in ("fmt", "STUBS", *LAMMPS_PACKAGES)))
+
+
+def pack_members(tree: Path) -> list[Path]:
+    """The files and folders of a full source tree that --pack-source keeps."""
+    members = [p for p in (tree / "src").iterdir() if p.is_file()]
+    members += [tree / d for d in PACK_DIRS] + [tree / "potentials" / n for n in POTENTIAL_FILES]
+    return members + [p for p in (tree / "LICENSE", tree / "README") if p.exists()]
 
 
 def pack_source(out: Path, echo=print) -> Path:
@@ -347,9 +356,7 @@ def pack_source(out: Path, echo=print) -> Path:
             tree, _ = fetch_source(work, log)
         check_source(tree)
         top = f"lammps-{DEBIAN_VERSION}"
-        members = [p for p in (tree / "src").iterdir() if p.is_file()]
-        members += [tree / d for d in PACK_DIRS] + [tree / "potentials" / n for n in POTENTIAL_FILES]
-        members += [p for p in (tree / "LICENSE", tree / "README") if p.exists()]
+        members = pack_members(tree)
         tmp_out = out.with_name(out.name + ".tmp")
         with tarfile.open(tmp_out, "w:xz") as tar:
             for m in members:
