@@ -81,7 +81,11 @@ class Session:
             sample: Callable[[float], bool | None] | None = None, thermo_every_ps: float = 1.0) -> float:
         """Run `duration_ps` as one logical LAMMPS run (ramps and fix deform span all of it)
         in chunks of `chunk_ps`; `sample(t_ps)` is called after each chunk, t from 0, and
-        ends the run early by returning True. Returns the time run [ps]."""
+        ends the run early by returning True. Returns the time run [ps].
+
+        A chunk that ends short (LAMMPS' `timer timeout` stopped it) ends the run too: its
+        last step is no thermo step, so no keyword that needs a compute (temp, press) is
+        read after it; `sample` is still called, with the time actually run."""
         total = self.steps(duration_ps)
         chunk = max(1, min(total, self.steps(chunk_ps)))
         start = int(self.lmp.get_thermo("step"))
@@ -91,8 +95,11 @@ class Session:
         while done < total:
             n = min(chunk, total - done)
             self.command(f"run {n} start {start} stop {stop} pre {'yes' if done == 0 else 'no'} post no")
-            done += n
+            planned, done = done + n, int(self.lmp.get_thermo("step")) - start
             stop_now = bool(sample(done * self.dt_ps)) if sample is not None else False
+            if done < planned:
+                progress(f"  {label}: stopped by the wall-time limit at {done * self.dt_ps:.2f} ps")
+                break
             tenth = int(10 * done / total)
             if tenth != last_report:
                 last_report = tenth
