@@ -15,12 +15,20 @@
 #   that sample, and this machine's build as a fallback.
 # There (the device tool, carry [".smtbq"]):
 #     bash benchmarks/md_smtbq_device.sh
-# Back in $OUT: build.txt, calibration.txt, smtbq.tar.gz, ma_1e9.tar.gz, ma_1e8.tar.gz,
-# log.txt. Unpack and analyse here: docs/oxide.md, "Device run".
+# Back in $OUT: build.txt, calibration.txt, smtbq.tar.gz, smtbq_fallback.tar.gz, ma_1e9.tar.gz,
+# ma_1e8.tar.gz, log.txt. Unpack and analyse here: docs/oxide.md, "Device run".
 set -u
 MODE=${1:-run}
-SMTBQ_RANKS=${SMTBQ_RANKS:-8}
+# SMTB-Q on two rank counts at once: on 2026-12-21 the 8-rank run died with a segmentation fault
+# 60-80 steps into its 5000 K anneal (2x2x2 subdomains of 8 x 8 x 7 A under a 14.2 A ghost
+# cutoff), where 2 ranks ran 200 steps of the same trajectory on the 2-core machine. The
+# first rank count's result is the one read; the second is the fallback.
+SMTBQ_RANKS=${SMTBQ_RANKS:-4}
+SMTBQ_FALLBACK_RANKS=${SMTBQ_FALLBACK_RANKS:-2}
 MA_RANKS=${MA_RANKS:-4}
+# the melt's cost per atom-step against the calibration's (crystal density, 3000 K): 2270
+# against 4840 atom-steps/s on 8 ranks on 2026-12-21 (the device's log.txt)
+MELT_SPEED=${MELT_SPEED:-0.47}
 BUDGET_S=${BUDGET_S:-520}        # the whole call, from its start
 
 if [ "$MODE" = pack ]; then
@@ -61,16 +69,16 @@ if ! $WS lammps-build --source .smtbq/lammps-src.tar.xz --jobs "$(nproc)" > "$OU
 fi
 cat "$OUT/build.txt"; cat "$WARP_SPRAY_LAMMPS_DIR/build-info.json" >> "$OUT/build.txt" 2>/dev/null
 
-echo "== 2. SMTB-Q calibration, $SMTBQ_RANKS ranks ($(left) s left)"
-mpirun -np "$SMTBQ_RANKS" python3 benchmarks/bench_smtbq.py --cells 3 3 4 --steps 30 --qeq 10:1e-4 > "$OUT/calibration.txt" 2>&1
+echo "== 2. SMTB-Q calibration, $SMTBQ_FALLBACK_RANKS ranks: the slower run sets the stage lengths ($(left) s left)"
+mpirun -np "$SMTBQ_FALLBACK_RANKS" python3 benchmarks/bench_smtbq.py --cells 3 3 4 --steps 30 --qeq 10:1e-4 > "$OUT/calibration.txt" 2>&1
 cat "$OUT/calibration.txt"
 RATE=$(sed -n 's/^rate=\([0-9.e+]*\) .*/\1/p' "$OUT/calibration.txt")
 RUN_S=$(( $(left) - 40 ))
 # the scenario's MD is 9.2 ps at 1 fs (9200 steps of 216 atoms); keep 30 % of the time for
 # start-up, minimisations, analysis; scale every stage by f <= 1
-SETS=$(python3 - "$RATE" "$RUN_S" <<'EOF'
+SETS=$(python3 - "$RATE" "$RUN_S" "$MELT_SPEED" <<'EOF'
 import sys
-rate, run_s = float(sys.argv[1] or 0), float(sys.argv[2])
+rate, run_s = float(sys.argv[1] or 0) * float(sys.argv[3]), float(sys.argv[2])
 f = max(0.1, min(1.0, 0.7 * rate * run_s / 216 / 9200))
 keys = {"quench.anneal_ps": f"[{2.0 * f:.4g}]", "quench.compress_ps": 1.0 * f, "quench.equilibrate_melt_ps": 0.5 * f,
         "quench.cooling_rate_K_ps": f"[{2350.0 / f:.6g}]", "quench.equilibrate_final_ps": 1.0 * f,
@@ -89,12 +97,15 @@ guard() {  # SIGINT 25 s before the budget ends (finished stages stay on disk); 
 MA="oxide-rates pull .smtbq/ma --set potential.lammps=build"
 guard mpirun -np "$SMTBQ_RANKS" $WS oxide scenarios/oxide-smtbq.toml --out /tmp/smtbq ${SETS#scale=* } > /tmp/smtbq.log 2>&1 &
 P1=$!
+guard mpirun -np "$SMTBQ_FALLBACK_RANKS" $WS oxide scenarios/oxide-smtbq.toml --out /tmp/smtbq_fallback ${SETS#scale=* } \
+  > /tmp/smtbq_fallback.log 2>&1 &
+P4=$!
 guard mpirun -np "$MA_RANKS" $WS $MA --rates 1e9 --max-strain 0.13 --out /tmp/ma_1e9 --wall-limit-s $(( $(left) - 75 )) > /tmp/ma_1e9.log 2>&1 &
 P2=$!
 guard mpirun -np "$MA_RANKS" $WS $MA --rates 1e8 --max-strain 0.022 --out /tmp/ma_1e8 --wall-limit-s $(( $(left) - 75 )) > /tmp/ma_1e8.log 2>&1 &
 P3=$!
-wait $P1 $P2 $P3   # not a bare `wait`: it would wait for the tee of the log too
-for j in smtbq ma_1e9 ma_1e8; do
+wait $P1 $P2 $P3 $P4   # not a bare `wait`: it would wait for the tee of the log too
+for j in smtbq smtbq_fallback ma_1e9 ma_1e8; do
   echo "-- $j"; tail -12 /tmp/$j.log; cp /tmp/$j.log /tmp/$j/ 2>/dev/null
   tar -czf "$OUT/$j.tar.gz" -C /tmp "$j" 2>/dev/null
 done
