@@ -20,6 +20,7 @@
 #                and with the film) at 200 cells/d_p, for the bonded area's convergence
 #   fixed200:    every 200 cells/d_p probe of bound and bound200 again after the supports' fix of
 #                ef5e3d6 (the fixed bottom one node plane low at 30 um, 200 cells/d_p)
+#   bound300:    the bound's probes for Ti-6Al-4V bare at 300 cells/d_p, 400-650 m/s
 # Back in $OUT: gpu.txt, adhesion.log, one folder per search with its vcrit.json (probes'
 # result.h5 files stay on the machine), summary.md (python -m benchmarks.adhesion_table), and
 # probes.md: every search's and scan's probes with their bonded area, adhesion work per bonded
@@ -113,6 +114,11 @@ elif [ "$plan" = fixed200 ]; then   # every 200 cells/d_p probe again after the 
   for v in 500 550 590 620 670 740; do probe cpti-200-fixed/v-$v $C $v "${U[@]}" "${c200[@]}"; done
   probe ti64-bilinear-200-fixed/v-900 $B 900 "${c200[@]}"
   probe ti64-film-bilinear-200-fixed/v-900 $BF 900 "${c200[@]}"
+elif [ "$plan" = bound300 ]; then   # does the bound's fall go on past 200 cells/d_p (h = 0.1 um, below
+  U=(--set adhesion.separation_law=unbreakable)   # Ti-6Al-4V's 0.17 um thermal length over 10 ns)?
+  for v in 400 450 500 550 600 650; do
+    probe ti64-300/v-$v $B $v "${U[@]}" --set numerics.cells_per_diameter=300
+  done
 fi
 wait
 python3 -m benchmarks.adhesion_table "$OUT/searches" > "$OUT/summary.md" 2>> "$log"
