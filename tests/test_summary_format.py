@@ -7,9 +7,13 @@ from types import SimpleNamespace
 from warp_spray.summary import format_summary
 
 
-def _print(summary, damage=False, separation_law="bilinear"):
-    scn = SimpleNamespace(name="t", projectile=SimpleNamespace(material=SimpleNamespace(name="CP-Ti"),
+def _print(summary, damage=False, separation_law="bilinear", target_melt_K=None):
+    target = SimpleNamespace(material=None if target_melt_K is None else
+                             SimpleNamespace(name="Ti-6Al-4V", melt_temperature_K=target_melt_K))
+    scn = SimpleNamespace(name="t", projectile=SimpleNamespace(material=SimpleNamespace(name="CP-Ti",
+                                                                                        melt_temperature_K=1933.0),
                                                                diameter_um=30.0, velocity_m_s=900.0, shape="sphere"),
+                          target=target,
                           numerics=SimpleNamespace(geometry="axisymmetric"), cells_across_diameter=lambda: 12.0,
                           damage=SimpleNamespace(enabled=damage),
                           adhesion=SimpleNamespace(enabled=True, separation_law=separation_law))
@@ -73,3 +77,15 @@ def test_books_that_do_not_close_are_a_warning():
     warning = [x for x in suspect if x.startswith("  warning:")]
     assert len(warning) == 1 and "5.3 % of the initial kinetic energy is unaccounted" in warning[0]
     assert "numerically suspect" in warning[0]
+
+
+def test_a_temperature_at_the_melting_point_is_a_warning():
+    """The model has no melting: a run whose hottest point reached the lower T_melt of the two
+    bodies says so (CP-Ti at 45 deg, d_p/50: 1959 K against 1933 K); below it, or with no
+    temperature in the summary, nothing is said."""
+    assert not any("melting" in x for x in _print({"max_temperature_K": 1932.0}))
+    assert not any("melting" in x for x in _print({}))
+    hot = [x for x in _print({"max_temperature_K": 1959.4}) if x.startswith("  warning:")]
+    assert len(hot) == 1 and "1959 K" in hot[0] and "CP-Ti's melting temperature (1933 K)" in hot[0]
+    lower = [x for x in _print({"max_temperature_K": 1900.0}, target_melt_K=1850.0) if "melting" in x]
+    assert len(lower) == 1 and "Ti-6Al-4V's melting temperature (1850 K)" in lower[0]

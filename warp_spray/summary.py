@@ -117,6 +117,23 @@ def books_warning(energy_error: float) -> str | None:
             f"unaccounted for (a sound run: under {100 * BOOKS_TOLERANCE:g} %); the result is numerically suspect")
 
 
+def melt_warning(scn, s: dict) -> str | None:
+    """A warning when some point reached the lower melting temperature of the two bodies, else
+    None. The model has no melting: no latent heat, and the bilinear Johnson-Cook flow stress
+    (study eq. 1-2) is zero at and above T_melt, so such material is a strengthless solid, not
+    a melt (seen at oblique impacts on the d_p/50 grid, docs/angle.md)."""
+    bodies = [m for m in (scn.projectile.material, getattr(scn.target, "material", None)) if m is not None]
+    t_max = s.get("max_temperature_K")
+    if t_max is None or not bodies:
+        return None
+    first = min(bodies, key=lambda m: m.melt_temperature_K)
+    if t_max < first.melt_temperature_K:
+        return None
+    return (f"the temperature reached {t_max:.0f} K, at or above {first.name}'s melting temperature "
+            f"({first.melt_temperature_K:.0f} K): the model has no melting (no latent heat, zero strength "
+            "above it), so that material is outside what it represents")
+
+
 def bound_words(scn) -> str:
     """Says so when the outcome is the formation-limited bound's, not the model's prediction."""
     if scn.adhesion.enabled and scn.adhesion.separation_law == "unbreakable":
@@ -155,9 +172,9 @@ def format_summary(scn, res) -> str:
         lines.append(f"    {'ejected + eroded points':<24} {gone:12.2f} nJ  {100 * gone / e0:6.2f} %  (kinetic + internal: "
                      "part of the above)")
     lines.append(f"    {'unaccounted (time int.)':<24} {'':>12}     {100 * s['energy_error']:6.2f} %")
-    warning = books_warning(s["energy_error"])
-    if warning:
-        lines.append(f"  warning: {warning}")
+    for warning in (books_warning(s["energy_error"]), melt_warning(scn, s)):
+        if warning:
+            lines.append(f"  warning: {warning}")
     lines.append(f"  {s['n_particles']} material points, {s['steps']} steps, {s['wall_time_s']:.1f} s wall on {s['device']}")
     if res.result_path:
         lines.append(f"  result: {res.result_path}")
