@@ -167,8 +167,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     device = start_device(args.device or scn.numerics.device)
     from warp_spray.memory_estimate import refuse_if_too_big
 
-    refuse_if_too_big(scn, device)  # from the counts, before a point is placed
+    need = refuse_if_too_big(scn, device)  # from the counts, before a point is placed
     out = args.out or Path("results") / scn.name
+    if not args.resume:  # a resumed run has written part of its outputs already
+        from warp_spray.disk_estimate import refuse_if_disk_short
+
+        refuse_if_disk_short([(scn, need.n_points)], out)
     from warp_spray.driver import RunOptions, run_scenario
     from warp_spray.summary import format_summary
 

@@ -152,7 +152,6 @@ def run_sweeps(specs: list[SweepSpec], out_root: Path, *, scheduler: str | None 
     outcomes, jobs = [], []
     for spec in specs:
         out = Path(out_root) / spec.name
-        _write_sweep_record(spec, out)
         oc = SweepOutcome(spec, out)
         for case in spec.cases:
             if same_scenario(out / case.name / RESULT, case.scenario):
@@ -164,6 +163,13 @@ def run_sweeps(specs: list[SweepSpec], out_root: Path, *, scheduler: str | None 
         for oc in outcomes:
             print(f"sweep {oc.spec.name}: {len(oc.spec.cases)} cases, {len(oc.reused)} already complete "
                   f"-> {oc.out_dir}", file=sys.stderr)
+    if jobs:  # every case's outputs stay: they must fit together, whatever runs at once
+        from warp_spray.disk_estimate import refuse_if_disk_short
+        from warp_spray.memory_estimate import estimate
+
+        refuse_if_disk_short([(case.scenario, estimate(case.scenario).n_points) for _, case in jobs], Path(out_root))
+    for oc in outcomes:
+        _write_sweep_record(oc.spec, oc.out_dir)
     try:
         if jobs:
             _run_on_cluster(jobs, specs, scheduler, device, workers, workers_per_gpu, progress)
