@@ -44,7 +44,7 @@ def test_a_run_that_cannot_fit_is_refused_before_anything_is_written(tmp_path, m
             *[a for s in SMALL for a in ("--set", s)]]
     assert cli.main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "output.snapshot_every" in err[0] and "GiB free under" in err[0]
+    assert len(err) == 1 and "output.snapshot_every: this run's outputs" in err[0] and "GiB free under" in err[0]
     assert not out.exists()
 
 
@@ -57,5 +57,5 @@ def test_a_sweep_that_cannot_fit_is_refused_before_anything_is_written(tmp_path,
     out = tmp_path / "sweeps"
     assert cli.main(["sweep", str(sweep), "--out", str(out), "--device", "cpu", "--quiet"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "these runs' outputs" in err[0] and "per case" in err[0]
+    assert len(err) == 1 and "these 2 runs' outputs" in err[0] and "(the largest: " in err[0]
     assert not any(out.rglob("*"))   # the output folder is made first; nothing is written in it

@@ -82,10 +82,11 @@ def refuse_if_disk_short(runs: list[tuple[object, int]], out_dir: Path) -> int:
     free = free_bytes(out_dir)
     if need <= USABLE_FRACTION * free:
         return need
-    scn = runs[0][0]
-    what = "these runs' outputs" if len(runs) > 1 else "this run's outputs"
+    scn, n = max(runs, key=lambda r: output_bytes(*r))
+    what = (f"these {len(runs)} runs' outputs need up to {need / 2**30:.1f} GiB (the largest: "
+            if len(runs) > 1 else f"this run's outputs need up to {need / 2**30:.1f} GiB (")
     raise ScenarioError(
-        f"output.snapshot_every: {what} need up to {need / 2**30:.1f} GiB ({snapshot_count(scn)} snapshots of "
-        f"{runs[0][1]:,} material points{' per case' if len(runs) > 1 else ''}, with checkpoints), "
-        f"{free / 2**30:.1f} GiB free under {out_dir}: raise output.snapshot_every (snapshots are taken at t = 0, "
-        f"every snapshot_every-th output and the last), lower numerics.cells_per_diameter, or free space")
+        f"output.snapshot_every: {what}{snapshot_count(scn)} snapshots of {n:,} material points and its "
+        f"checkpoints), {free / 2**30:.1f} GiB free under {out_dir}: raise output.snapshot_every (snapshots are "
+        f"taken at t = 0, every snapshot_every-th output and the last), lower numerics.cells_per_diameter, "
+        f"or free space")
