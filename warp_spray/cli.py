@@ -171,7 +171,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     out = args.out or Path("results") / scn.name
     if not args.resume:  # a resumed run has written part of its outputs already
         from warp_spray.disk_estimate import refuse_if_disk_short
+        from warp_spray.io.outdir import check_output_path
 
+        check_output_path(out)  # a --out that is a file is named as such, not as a full disk
         refuse_if_disk_short([(scn, need.n_points)], out)
     from warp_spray.driver import RunOptions, run_scenario
     from warp_spray.summary import format_summary

@@ -66,12 +66,15 @@ def output_bytes(scn, n_points: int) -> int:
     return snaps + ckpt
 
 
-def free_bytes(out_dir: Path) -> int:
-    """Free bytes on the disk that holds out_dir (or its nearest existing parent)."""
+def free_bytes(out_dir: Path) -> int | None:
+    """Free bytes on the disk that holds out_dir (or its nearest existing parent); None where
+    the file system reports no capacity at all (sysfs, procfs: nothing can be written there,
+    and the output folder's own check says so)."""
     p = Path(out_dir).resolve()
     while not p.exists():
         p = p.parent
-    return shutil.disk_usage(p).free
+    usage = shutil.disk_usage(p)
+    return usage.free if usage.total > 0 else None
 
 
 def refuse_if_disk_short(runs: list[tuple[object, int]], out_dir: Path) -> int:
@@ -80,7 +83,7 @@ def refuse_if_disk_short(runs: list[tuple[object, int]], out_dir: Path) -> int:
     estimate [bytes]."""
     need = sum(output_bytes(scn, n) for scn, n in runs)
     free = free_bytes(out_dir)
-    if need <= USABLE_FRACTION * free:
+    if free is None or need <= USABLE_FRACTION * free:
         return need
     scn, n = max(runs, key=lambda r: output_bytes(*r))
     what = (f"these {len(runs)} runs' outputs need up to {need / 2**30:.1f} GiB (the largest: "
