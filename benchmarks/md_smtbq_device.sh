@@ -21,10 +21,11 @@ set -u
 MODE=${1:-run}
 # SMTB-Q on two rank counts at once: on 2026-12-21 the 8-rank run died with a segmentation fault
 # 60-80 steps into its 5000 K anneal (2x2x2 subdomains of 8 x 8 x 7 A under a 14.2 A ghost
-# cutoff), where 2 ranks ran 200 steps of the same trajectory on the 2-core machine. The
-# first rank count's result is the one read; the second is the fallback.
-SMTBQ_RANKS=${SMTBQ_RANKS:-4}
-SMTBQ_FALLBACK_RANKS=${SMTBQ_FALLBACK_RANKS:-2}
+# cutoff), and 4 ranks died the same way at steps 80-100 on the 2-core machine, where 2 ranks
+# ran 200 steps of the same trajectory. The first rank count's result is the one read; the
+# second (serial: no domain decomposition at all) is the fallback.
+SMTBQ_RANKS=${SMTBQ_RANKS:-2}
+SMTBQ_FALLBACK_RANKS=${SMTBQ_FALLBACK_RANKS:-1}
 MA_RANKS=${MA_RANKS:-4}
 # the melt's cost per atom-step against the calibration's (crystal density, 3000 K): 2270
 # against 4840 atom-steps/s on 8 ranks on 2026-12-21 (the device's log.txt)
