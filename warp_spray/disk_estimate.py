@@ -81,11 +81,12 @@ def refuse_if_disk_short(runs: list[tuple[object, int]], out_dir: Path) -> int:
     """Raise ScenarioError (exit 2, one line) when the outputs of ``runs`` ((scenario, material
     points) pairs, all written under out_dir) do not fit in what is free there. Returns the
     estimate [bytes]."""
-    need = sum(output_bytes(scn, n) for scn, n in runs)
+    sizes = [output_bytes(scn, n) for scn, n in runs]
+    need = sum(sizes)
     free = free_bytes(out_dir)
     if free is None or need <= USABLE_FRACTION * free:
         return need
-    scn, n = max(runs, key=lambda r: output_bytes(*r))
+    scn, n = runs[sizes.index(max(sizes))]
     what = (f"these {len(runs)} runs' outputs need up to {need / 2**30:.1f} GiB (the largest: "
             if len(runs) > 1 else f"this run's outputs need up to {need / 2**30:.1f} GiB (")
     raise ScenarioError(
